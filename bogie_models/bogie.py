@@ -56,7 +56,12 @@ from exudyn.itemInterface import (
     ObjectRotationalMass1D,
 )
 
-from bogie_models.element import ContactElement, ContactHandles, add_contact_element, element_force
+from bogie_models.element import (
+    ContactElement,
+    ContactHandles,
+    add_contact_element,
+    element_force_entry,
+)
 from bogie_models.params import (
     ConstantSpeed,
     FreeRunning,
@@ -224,9 +229,10 @@ class AxleWheelContact(ContactElement):
 
     def user_function(self):
         element = self
+        force = element_force_entry()
 
         def contact_force(mbs, t, itemNumber, q, q_t):
-            fx, fy, mz = element_force(t, q[0], q[1], q[3], q_t[0], q_t[1], q_t[3], element.blob)
+            fx, fy, mz = force(t, q[0], q[1], q[3], q_t[0], q_t[1], q_t[3], element.blob)
             return [fx, fy, 0.0, mz]
 
         return contact_force

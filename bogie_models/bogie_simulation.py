@@ -524,7 +524,7 @@ class BogieSimulation:
         sd.SetODE2Coordinates(q.tolist(), configuration=exu.ConfigurationType.Initial)
         sd.SetODE2Coordinates_t(v.tolist(), configuration=exu.ConfigurationType.Initial)
         for slot, phi in zip(self.model.wheels, state.contact_angles, strict=True):
-            slot.contact.element.set_warm_angle(phi)
+            slot.contact.element.set_warm_angle(phi, q[self._wheel_rotation_index(slot)])
 
     def constrained_coordinates(self, rotations: bool = False) -> list[int]:
         """Coordinates held by the guidance (frame x if guided) and, optionally, all wheel

@@ -42,9 +42,49 @@ from dataclasses import dataclass
 import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import ObjectGenericODE2
-from numba import njit
+from numba import njit, types
 
 from contact.kernel import NOUT, OUT_FX, OUT_FY, OUT_MZ, contact_kernel
+
+#: numba types of the element functions' arguments (:func:`direct_entry`)
+FLOAT_TYPE = types.float64
+ARRAY_TYPE = types.Array(types.float64, 1, "C")
+
+
+def direct_entry(dispatcher, *arg_types):
+    """The compiled entry point of a numba function for one signature.
+
+    Calling it skips numba's type dispatch, which for the eight arguments of
+    :func:`element_force` costs more than the call itself (measured: 0.68 us a call
+    through the dispatcher, 0.24 us through the entry point, 0.14 us for an empty
+    Python function).  The caller must pass exactly these types (the Exudyn user
+    functions do: Python floats and the element's float64 blob); the disk cache of
+    the dispatcher is used as for an ordinary call.
+
+    Parameters
+    ----------
+    dispatcher : numba.core.registry.CPUDispatcher
+        An ``@njit`` function.
+    *arg_types : numba.types.Type
+        Its argument types.
+    """
+    return dispatcher.compile(tuple(arg_types))
+
+
+def warm_angle(phi: float, theta: float) -> float:
+    """The kernel's warm start (``warm[0]`` of :func:`contact.kernel.contact_kernel`):
+    the spatial angle ``phi + theta`` in [-pi, pi) of the material angle ``phi`` at
+    rotation ``theta`` [rad]; NaN stays NaN (start below the centre)."""
+    a = float(phi) + float(theta)
+    if not math.isfinite(a):
+        return math.nan
+    return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+
+
+def element_force_entry():
+    """:func:`element_force` without type dispatch (:func:`direct_entry`)."""
+    return direct_entry(element_force, *([FLOAT_TYPE] * 7), ARRAY_TYPE)
+
 
 # -- blob layout -------------------------------------------------------------------------
 _N_WHEEL, _N_HARM, _N_SPL, _N_PAR = 0, 1, 2, 3
@@ -223,13 +263,15 @@ class ContactElement:
         self.kernel.set_radius(radius)
         self.blob = self._pack()
 
-    def set_warm_angle(self, phi: float) -> None:
-        """Warm start of the contact search (material angle [rad]; NaN: below the centre).
+    def set_warm_angle(self, phi: float, theta: float = 0.0) -> None:
+        """Warm start of the contact search: material angle ``phi`` at wheel rotation
+        ``theta`` [rad] (NaN: below the centre).
 
-        Also requests a global scan at the next call (the kernel's ``warm[1]`` flag),
-        so that a run starts on the right contact point of a non-convex pair.
+        Stored as the kernel's spatial warm angle (:func:`warm_angle`).  Also requests
+        a global scan at the next call (the kernel's ``warm[1]`` flag), so that a run
+        starts on the right contact point of a non-convex pair.
         """
-        self.blob[_WARM] = float(phi)
+        self.blob[_WARM] = warm_angle(phi, theta)
         self.blob[_WARM + 1] = 1.0
 
     # -- evaluation --------------------------------------------------------------------
@@ -269,9 +311,10 @@ class ContactElement:
     def user_function(self):
         """The ``forceUserFunction(mbs, t, itemNumber, q, q_t)`` for Exudyn."""
         element = self
+        force = element_force_entry()
 
         def contact_force(mbs, t, itemNumber, q, q_t):
-            return element_force(t, *q, *q_t, element.blob)
+            return force(t, *q, *q_t, element.blob)
 
         return contact_force
 

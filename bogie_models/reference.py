@@ -132,7 +132,7 @@ class ReferenceModel:
         if t_eval is None:
             t_eval = np.linspace(0.0, duration, round(duration / 1e-4) + 1)
         t_eval = np.clip(np.asarray(t_eval, dtype=float), 0.0, duration)
-        self.element.set_warm_angle(initial.contact_angle)
+        self.element.set_warm_angle(initial.contact_angle, initial.wheel_q[2])
         y0 = self.initial_vector(initial)
         t0 = time.perf_counter()
         sol = solve_ivp(

@@ -438,7 +438,7 @@ class Simulation:
             q, v = self._track_start(q, v, initial, duration)
         self.mbs.systemData.SetODE2Coordinates(q, configuration=exu.ConfigurationType.Initial)
         self.mbs.systemData.SetODE2Coordinates_t(v, configuration=exu.ConfigurationType.Initial)
-        self.element.set_warm_angle(initial.contact_angle)
+        self.element.set_warm_angle(initial.contact_angle, initial.wheel_q[2])
         ss = simulation_settings(duration, solver)
         t0 = time.perf_counter()
         try:

@@ -84,7 +84,14 @@ import scipy.sparse as sp
 from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2, SensorNode
 from numba import njit
 
-from bogie_models.element import kernel_array_block, unpack_kernel_arrays
+from bogie_models.element import (
+    ARRAY_TYPE,
+    FLOAT_TYPE,
+    direct_entry,
+    kernel_array_block,
+    unpack_kernel_arrays,
+    warm_angle,
+)
 from bogie_models.results import EnergyBalance, cumulative_integral
 from bogie_models.track_fe import (
     ModalTrack,
@@ -653,10 +660,11 @@ class TrackContact:
         self.kernel.set_radius(radius)
         self.blob = self._pack()
 
-    def set_warm_angle(self, phi: float) -> None:
-        """Warm start of the contact search (material angle [rad]; NaN: below the centre)
-        and a global scan at the next call (as :meth:`ContactElement.set_warm_angle`)."""
-        self.blob[_B_WARM] = float(phi)
+    def set_warm_angle(self, phi: float, theta: float = 0.0) -> None:
+        """Warm start of the contact search (material angle ``phi`` at rotation ``theta``
+        [rad]; NaN: below the centre) and a global scan at the next call (as
+        :meth:`ContactElement.set_warm_angle`)."""
+        self.blob[_B_WARM] = warm_angle(phi, theta)
         self.blob[_B_WARM + 1] = 1.0
         self.blob[_B_XOFF] = 0.0
 
@@ -739,11 +747,12 @@ class TrackContact:
         n = f.size
         fromiter = np.fromiter
         f64 = np.float64
+        force = direct_entry(
+            coupled_contact_force, FLOAT_TYPE, ARRAY_TYPE, ARRAY_TYPE, ARRAY_TYPE, ARRAY_TYPE
+        )
 
         def contact_force(mbs, t, itemNumber, q, q_t):
-            return coupled_contact_force(
-                t, fromiter(q, f64, n), fromiter(q_t, f64, n), element.blob, f
-            )
+            return force(t, fromiter(q, f64, n), fromiter(q_t, f64, n), element.blob, f)
 
         return contact_force
 

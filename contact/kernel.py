@@ -86,7 +86,7 @@ from numba import njit
 
 from contact import geometry as _geometry
 from contact._jit import rail_eval, wheel_eval
-from contact.geometry import find_patches
+from contact.geometry import _wrap_pi, find_patches
 from contact.laws import (
     NPARAM,
     P_C11,
@@ -215,8 +215,12 @@ def contact_kernel(q, wc, dphi, R0, rk, ra, rp, rx0, rdx, rc, params, warm, out)
     params : float64[NPARAM]
         :meth:`contact.laws.ContactLaws.to_array` (layout in :mod:`contact.laws`).
     warm : float64[2], in/out
-        ``warm[0]``: last contact angle (warm start; NaN: start below the centre,
-        ``-theta``); receives the new one.  ``warm[1]``: scan flag -- if non-zero a
+        ``warm[0]``: spatial angle ``psi = phi + theta`` of the last contact point,
+        in [-pi, pi) (warm start; NaN: start below the centre, ``psi = 0``); receives
+        the new one.  Spatial, not material: between two calls the wheel turns by
+        ``omega dt`` (3e-3 rad for half an RK44 stage at 100 km/h) while the contact
+        point stays near the bottom, so the spatial angle is the closer start and
+        Newton needs fewer iterations.  ``warm[1]``: scan flag -- if non-zero a
         scan of the window runs in this call whatever the gate says (density of the
         gate or ``params[P_N_SCAN]``, or the search's default count) and the flag is
         reset to 0.
@@ -242,9 +246,10 @@ def contact_kernel(q, wc, dphi, R0, rk, ra, rp, rx0, rdx, rc, params, warm, out)
     th = q[2]
     hw = params[P_HALF_WINDOW]
     n_scan = int(params[P_N_SCAN])
-    guess = warm[0]
-    if not math.isfinite(guess):
-        guess = -th
+    psi_w = warm[0]
+    if not math.isfinite(psi_w):
+        psi_w = 0.0
+    guess = psi_w - th
     force = warm[1] != 0.0
     warm[1] = 0.0
     minima = np.empty((MAX_CONTACTS, 2))
@@ -269,7 +274,7 @@ def contact_kernel(q, wc, dphi, R0, rk, ra, rp, rx0, rdx, rc, params, warm, out)
         force,
         minima,
     )
-    warm[0] = phi_c
+    warm[0] = _wrap_pi(phi_c + th)
     if n_min <= 0:
         # no interior minimum in the window: the edge point stands in for the contact
         minima[0, 0] = phi_c
