@@ -6,7 +6,10 @@ Kalker-SHE creep, order-20 polygon of 0.1 mm, 100 km/h, constant-speed guidance
 
 1. Cost per RK44 step (h = 1e-4 s) of the wheel model vs. the same model with the
    contact replaced by a linear spring-damper (``CoordinateSpringDamper``, the floor),
-   and where the difference goes: Exudyn -> Python callback, numba dispatch, kernel.
+   and where the difference goes.  Two more variants split it: the contact element
+   with an empty Python body (what Exudyn's four callbacks a step cost by themselves)
+   and with a linear spring through the element's compiled call path (what any
+   compiled contact law costs before its first line).
 2. Wall time for 1 s simulated vs. SciPy ``solve_ivp`` on the same equations and
    kernel, at equal accuracy (max normal-force error <= 0.5 % of the static load
    against a DOP853 rtol 1e-10 reference): the fastest SciPy setting that reaches it.
@@ -30,7 +33,7 @@ import numpy as np
 from exudyn.itemInterface import CoordinateSpringDamper, ObjectGenericODE2, SensorNode
 from numba import njit
 
-from bogie_models.element import element_force
+from bogie_models.element import ARRAY_TYPE, FLOAT_TYPE, direct_entry, element_force
 from bogie_models.params import ConstantSpeed, SolverSettings, prototype_single_wheel
 from bogie_models.reference import ReferenceModel
 from bogie_models.simulation import Simulation
@@ -97,9 +100,11 @@ def build_variant(variant: str, params, kernel, eq):
                 return (0.0, f if f > 0.0 else 0.0, 0.0)
 
         elif variant == "numba":
+            # the element's own call path (bogie_models.element.element_force_entry)
+            spring = direct_entry(_spring_in_numba, *([FLOAT_TYPE] * 7), ARRAY_TYPE)
 
             def uf(mbs, t, i, q, q_t):
-                return _spring_in_numba(t, *q, *q_t, blob)
+                return spring(t, *q, *q_t, blob)
 
         else:
             raise ValueError(variant)
@@ -130,12 +135,12 @@ def time_variant(mbs, duration: float, repeats: int) -> float:
     ss.timeIntegration.explicit.computeEndOfStepAccelerations = False
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = H
-    best = np.inf
+    walls = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
-        best = min(best, time.perf_counter() - t0)
-    return best / (duration / H)
+        walls.append(time.perf_counter() - t0)
+    return float(np.median(walls)) / (duration / H)
 
 
 def step_costs(duration: float, repeats: int) -> dict:
@@ -144,15 +149,20 @@ def step_costs(duration: float, repeats: int) -> dict:
     eq = sim.equilibrium()
     costs = {}
     keep = []
+    models = {}
     for variant in ("floor", "python", "numba"):
         sc, mbs = build_variant(variant, params, kernel, eq)
         keep.append(sc)
-        costs[variant] = time_variant(mbs, duration, repeats)
-    best = np.inf
+        models[variant] = mbs
+    sim.run(0.01)  # compile and warm up
+    walls = {k: [] for k in (*models, "wheel")}
+    # interleaved, so that a change of the machine's load hits all variants alike
     for _ in range(repeats):
+        for variant, mbs in models.items():
+            walls[variant].append(time_variant(mbs, duration, 1))
         r = sim.run(duration)
-        best = min(best, r.wall_time / r.steps)
-    costs["wheel"] = best
+        walls["wheel"].append(r.wall_time / r.steps)
+    costs = {k: float(np.median(v)) for k, v in walls.items()}
     # the kernel alone, compiled loop over the stored states (one call per state)
     Q = np.ascontiguousarray(np.c_[r.wheel_q, r.wheel_v, np.zeros((r.t.size, 2))])  # track frame
     out = np.zeros((Q.shape[0], 16))
@@ -191,47 +201,69 @@ def scipy_comparison(duration: float) -> dict:
     exudyn = []
     for solver in (
         SolverSettings(step=4e-4),
+        SolverSettings(step=3e-4),
         SolverSettings(step=2e-4),
         SolverSettings(step=1e-4),
         SolverSettings(
             method="DOPRI5", step=1e-3, relative_tolerance=1e-4, absolute_tolerance=1e-8
         ),
         SolverSettings(
+            method="DOPRI5", step=1e-3, relative_tolerance=3e-5, absolute_tolerance=3e-9
+        ),
+        SolverSettings(
             method="DOPRI5", step=1e-3, relative_tolerance=1e-5, absolute_tolerance=1e-9
         ),
     ):
         r = sim.run(duration, solver=solver)
-        d = {
-            "solver": solver.method,
-            "step": solver.step,
-            "rtol": solver.relative_tolerance if solver.method == "DOPRI5" else None,
-            "wall_s": r.wall_time,
-            "error": error(r.t, r.normal_force),
-        }
-        exudyn.append(d)
-    scipy = []
-    for method, rtol in (
-        ("RK23", 1e-4),
-        ("RK45", 3e-4),
-        ("RK45", 1e-4),
-        ("RK45", 1e-5),
-        ("LSODA", 1e-5),
-        ("DOP853", 1e-5),
-        ("DOP853", 1e-6),
-        ("LSODA", 1e-6),
-    ):
-        # dense output at the default run's times (1e-4 s), as the Exudyn sensors
-        sol = model.solve(
-            duration, eq.state, t_eval=default.t, method=method, rtol=rtol, atol=rtol * 1e-3
-        )
-        scipy.append(
+        exudyn.append(
             {
-                "method": method,
-                "rtol": rtol,
-                "wall_s": sol.wall_time,
-                "error": error(sol.t, sol.contact[:, 4]),
+                "solver": solver.method,
+                "step": solver.step,
+                "rtol": solver.relative_tolerance if solver.method == "DOPRI5" else None,
+                "walls_s": [r.wall_time],
+                "error": error(r.t, r.normal_force),
+                "run": (lambda solver=solver: sim.run(duration, solver=solver).wall_time),
             }
         )
+    scipy = []
+    # a ladder fine enough that the cheapest setting under 0.5 % is not a coin toss
+    # (RK45 at rtol 1e-4 lands within 1 % of the limit)
+    for method, rtols in (
+        ("RK23", (1e-4, 5e-5, 2e-5)),
+        ("RK45", (3e-4, 2e-4, 1e-4, 7e-5, 5e-5, 3e-5, 1e-5)),
+        ("LSODA", (1e-4, 3e-5, 1e-5, 3e-6, 1e-6)),
+        ("DOP853", (1e-4, 3e-5, 1e-5, 1e-6)),
+    ):
+        for rtol in rtols:
+
+            def solve(method=method, rtol=rtol):
+                # dense output at the default run's times (1e-4 s), as the Exudyn sensors
+                return model.solve(
+                    duration,
+                    eq.state,
+                    t_eval=default.t,
+                    method=method,
+                    rtol=rtol,
+                    atol=rtol * 1e-3,
+                )
+
+            sol = solve()
+            scipy.append(
+                {
+                    "method": method,
+                    "rtol": rtol,
+                    "walls_s": [sol.wall_time],
+                    "error": error(sol.t, sol.contact[:, 4]),
+                    "run": (lambda solve=solve: solve().wall_time),
+                }
+            )
+    # the settings that reach the accuracy are timed twice more: wall time = median of 3
+    for row in exudyn + scipy:
+        if row["error"] <= 0.005:
+            row["walls_s"] += [row["run"](), row["run"]()]
+    for row in exudyn + scipy:
+        del row["run"]
+        row["wall_s"] = float(np.median(row["walls_s"]))
 
     def cheapest(rows):
         ok = [r for r in rows if r["error"] <= 0.005]
@@ -295,8 +327,15 @@ def main(argv=None) -> dict:
     )
     print(
         f"breakdown of the wheel step over the floor [us]: Exudyn->Python callbacks "
-        f"{us['python'] - us['floor']:.2f}, numba dispatch {us['numba'] - us['python']:.2f}, "
+        f"{us['python'] - us['floor']:.2f}, compiled call {us['numba'] - us['python']:.2f}, "
         f"kernel {us['wheel'] - us['numba']:.2f} (4 calls of {us['kernel_call']:.2f})"
+    )
+    print(
+        f"ratios to the floor: wheel {costs['wheel'] / costs['floor']:.2f}, linear spring "
+        f"through the element's compiled path {costs['numba'] / costs['floor']:.2f}, empty "
+        f"Python callback {costs['python'] / costs['floor']:.2f} (the least any Python "
+        f"user-function contact can cost); wheel / compiled spring "
+        f"{costs['wheel'] / costs['numba']:.2f}"
     )
     print(f"equal accuracy (<= 0.5 %): Exudyn {cmp['exudyn_chosen']}")
     print(f"equal accuracy (<= 0.5 %): SciPy {cmp['scipy_chosen']}")
@@ -304,6 +343,9 @@ def main(argv=None) -> dict:
     print(f"memory of the long run: {mem}")
     result = {
         "step_cost_vs_floor_ratio": costs["wheel"] / costs["floor"],
+        "callback_vs_floor_ratio": costs["python"] / costs["floor"],
+        "spring_element_vs_floor_ratio": costs["numba"] / costs["floor"],
+        "step_cost_vs_spring_element_ratio": costs["wheel"] / costs["numba"],
         "speedup_vs_scipy": cmp["speedup"],
         "max_normal_force_error_vs_reference": cmp["default_error"],
         "peak_memory_mb": mem["peak_mb"],

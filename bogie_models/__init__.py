@@ -51,6 +51,7 @@ _EXPORTS = {
     "InitialState": "bogie_models.simulation",
     "Simulation": "bogie_models.simulation",
     "versions": "bogie_models.simulation",
+    "stable_solver": "bogie_models.simulation",
     "DivergenceError": "bogie_models.results",
     "WheelResult": "bogie_models.results",
     "Impacts": "bogie_models.results",

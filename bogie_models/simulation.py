@@ -155,6 +155,28 @@ def check_explicit_step(step: float, lam: float, what: str) -> None:
         )
 
 
+def stable_solver(lam: float, base: SolverSettings | None = None) -> SolverSettings:
+    """``base`` (default :meth:`SolverSettings.default`) with an RK44 step that is stable
+    for the fastest mode ``lam`` [1/s].
+
+    The step is divided by the smallest integer ``k`` with ``|lambda| h / k <=``
+    :data:`STABLE_STEP_FACTOR` (the limit of :func:`check_explicit_step`), so that the
+    stored samples stay on the grid of the base step; other methods are returned
+    unchanged.  Needed at low speed, where the creep damping ``~ 1/V`` makes the
+    longitudinal wheel modes fast (measured on the passenger bogie with 5 kN traction at
+    10 km/h: ``|lambda| = 1.68e4 1/s``, so h = 5e-5 s instead of 1e-4 s).
+    """
+    base = base or SolverSettings.default()
+    if base.method != "RK44":
+        return base
+    if not (math.isfinite(lam) and lam >= 0.0):
+        raise ParameterError(f"stable_solver: lam must be finite and >= 0, got {lam!r}")
+    k = max(1, math.ceil(lam * base.step / STABLE_STEP_FACTOR))
+    while lam * (base.step / k) > STABLE_STEP_FACTOR:  # rounding of the division
+        k += 1
+    return base if k == 1 else replace(base, step=base.step / k)
+
+
 def simulation_settings(duration: float, solver: SolverSettings) -> exu.SimulationSettings:
     """Exudyn settings of a headless run of ``duration`` with ``solver`` (no files, no output)."""
     ss = exu.SimulationSettings()

@@ -77,8 +77,8 @@ from wear.mapping import OperatingCondition
 R0 = 0.46  #: nominal wheel radius of the default bogie [m]
 FLAT_LENGTH = 0.03  #: rounded flat on the front wheel [m]
 TRACTION = 5000.0  #: creep force per wheel, both wheelsets driven [N]
-SWEEP_KMH = (40.0, 60.0, 80.0, 100.0, 120.0, 140.0, 160.0, 200.0, 250.0)
-QUICK_SWEEP_KMH = (40.0, 100.0, 200.0)
+SWEEP_KMH = (10.0, 15.0, 20.0, 40.0, 60.0, 80.0, 100.0, 120.0, 140.0, 160.0, 200.0, 250.0)
+QUICK_SWEEP_KMH = (10.0, 40.0, 100.0, 200.0)
 #: speed of the modal analysis (the modes barely depend on it: creep damping ~ 1/V)
 MODAL_KMH = 100.0
 MAX_ORDER = 80  #: orders recorded [-]
@@ -260,6 +260,13 @@ def peak_ratio(amplitude: np.ndarray) -> float:
     return float(a.max() / np.median(a))
 
 
+def rms_out_of_roundness(amplitude) -> float:
+    """RMS of the radius deviation from its mean, from the harmonic amplitudes ``A_n``
+    (orders 1, 2, ...): ``sqrt(sum A_n^2 / 2)`` (Parseval). [m]"""
+    a = np.asarray(amplitude, dtype=float)
+    return float(np.sqrt(0.5 * np.sum(a * a)))
+
+
 def case_numbers(history: WearHistory, speed_kmh: float) -> dict:
     """Growth, dominant order and spectra of the flat wheel (wheel 0) of one loop."""
     V = speed_kmh / 3.6
@@ -278,6 +285,7 @@ def case_numbers(history: WearHistory, speed_kmh: float) -> dict:
         "radius_loss_m": history.radius_loss[:, 0].tolist(),
         "peak_to_peak_m": np.ptp(history.values[:, 0, :], axis=1).tolist(),
         "peak_ratio": [peak_ratio(a) for a in amp],
+        "rms_m": [rms_out_of_roundness(a) for a in amp],
         "dominant_growing_order": dom.to_dict(),
         "growth_rate_per_km": fit.to_dict()["rate_per_km"],
         "growing_orders_share": float(np.mean(rates > 0.0)),
@@ -295,13 +303,26 @@ def growth_kind(numbers: Mapping) -> str:
     * ``"none"`` -- no order grows significantly (:func:`wear.growth.dominant_growing_order`);
     * ``"selective"`` -- a band grows while most orders decay: a polygonal pattern
       grows and the flat itself rounds off;
-    * ``"broadband"`` -- most orders grow: the defect deepens as a whole.
+    * ``"rounds off"`` -- most orders change alike and the RMS out-of-roundness
+      (:func:`rms_out_of_roundness`) falls: the flat gets shallower and longer, its
+      spectrum narrows towards the low orders (whose amplitudes may rise a little), and
+      no band takes over;
+    * ``"broadband"`` -- most orders grow and the RMS out-of-roundness rises: the
+      defect deepens as a whole.
 
-    "Most" is more than half of the orders (no tuned threshold).
+    "Most" is more than half of the orders (no tuned threshold).  ``"none"`` and
+    ``"rounds off"`` are the speeds where the flat does not grow (:data:`NOT_GROWING`).
     """
     if numbers["dominant_growing_order"]["order"] is None:
         return "none"
-    return "selective" if numbers["growing_orders_share"] < 0.5 else "broadband"
+    if numbers["growing_orders_share"] < 0.5:
+        return "selective"
+    rms = numbers["rms_m"]
+    return "rounds off" if rms[-1] < rms[0] else "broadband"
+
+
+#: Kinds of :func:`growth_kind` in which the flat does not grow.
+NOT_GROWING = ("none", "rounds off")
 
 
 def coverage(values, order: int | None, half_width: int = 3) -> float:
@@ -326,33 +347,34 @@ def choose_cases(rows: list[dict]) -> dict:
 
     ``polygon``: of the speeds with selective growth (:func:`growth_kind`), the one with
     the fastest dominant growth (any growing speed if none is selective).
-    ``contrast``: a speed without growth if the map has one (the one with the smallest
-    largest rate); otherwise the speed where the dominant order grows slowest, and
-    ``every_speed_grows`` is True -- the honest answer of the map.
+    ``contrast``: a speed where the flat does not grow (:data:`NOT_GROWING`) if the map
+    has one -- the one whose RMS out-of-roundness falls fastest; otherwise the speed
+    where the dominant order grows slowest, and ``every_speed_grows`` is True -- the
+    honest answer of the map.
     """
 
     def rate(r):
         v = r["dominant_growing_order"]["rate_per_km"]
         return -math.inf if v is None else v
 
-    def largest(r):
-        lo, hi = FIT_ORDERS
-        v = [x for x in r["growth_rate_per_km"][lo - 1 : hi] if x is not None]
-        return max(v) if v else -math.inf
+    def rms_change(r):
+        rms = r["rms_m"]
+        return rms[-1] / rms[0] if rms[0] > 0.0 else math.inf
 
     kinds = [r["growth_kind"] for r in rows]
     selective = [r for r in rows if r["growth_kind"] == "selective"]
-    growing = [r for r in rows if r["growth_kind"] != "none"]
-    none = [r for r in rows if r["growth_kind"] == "none"]
+    growing = [r for r in rows if r["growth_kind"] not in NOT_GROWING]
+    calm = [r for r in rows if r["growth_kind"] in NOT_GROWING]
     pool = selective or growing
     out = {
-        "every_speed_grows": not none,
+        "every_speed_grows": not calm,
         "kinds": dict(zip([f"{r['speed_kmh']:g}" for r in rows], kinds, strict=True)),
         "polygon": max(pool, key=rate)["speed_kmh"] if pool else None,
     }
-    if none:
-        out["contrast"] = min(none, key=largest)["speed_kmh"]
-        out["contrast_kind"] = "no growth"
+    if calm:
+        best = min(calm, key=rms_change)
+        out["contrast"] = best["speed_kmh"]
+        out["contrast_kind"] = f"no growth ({best['growth_kind']})"
     else:
         out["contrast"] = min(rows, key=rate)["speed_kmh"]
         out["contrast_kind"] = "slowest growth (no speed without growth in the map)"
@@ -435,10 +457,12 @@ def _cmap():
 
 
 def speed_map_figure(rows: list[dict], modes_hz: Mapping[str, float]):
-    """Growth rate per order over speed; dominant order and its frequency over speed."""
-    fig = _figure(1, 2, (13.0, 5.0))
-    ax_m = fig.add_subplot(1, 2, 1)
-    ax_f = fig.add_subplot(1, 2, 2)
+    """Growth rate per order over speed; dominant order and its frequency over speed;
+    the change of the RMS out-of-roundness over the map's mileage."""
+    fig = _figure(1, 3, (18.0, 5.0))
+    ax_m = fig.add_subplot(1, 3, 1)
+    ax_f = fig.add_subplot(1, 3, 2)
+    ax_r = fig.add_subplot(1, 3, 3)
     speeds = np.array([r["speed_kmh"] for r in rows])
     lo, hi = FIT_ORDERS
     orders = np.arange(lo, hi + 1)
@@ -453,7 +477,11 @@ def speed_map_figure(rows: list[dict], modes_hz: Mapping[str, float]):
     for name, f in modes_hz.items():
         n = order_of_frequency(f, vv / 3.6, R0)
         ax_m.plot(n, vv, styles.get(name, "k:"), lw=1.2, label=f"2 pi R0 f / V, {name} {f:.1f} Hz")
-    dom = [r["dominant_growing_order"]["order"] for r in rows]
+    # the dominant order only where the flat grows (growth_kind)
+    dom = [
+        r["dominant_growing_order"]["order"] if r["growth_kind"] not in NOT_GROWING else None
+        for r in rows
+    ]
     ax_m.plot(
         [d for d in dom if d],
         [v for v, d in zip(speeds, dom, strict=True) if d],
@@ -466,7 +494,10 @@ def speed_map_figure(rows: list[dict], modes_hz: Mapping[str, float]):
     ax_m.set_xlabel("order n [-]")
     ax_m.set_ylabel("speed [km/h]")
     ax_m.legend(fontsize=7, loc="upper right")
-    freq = [r["dominant_growing_order"]["frequency_Hz"] for r in rows]
+    freq = [
+        r["dominant_growing_order"]["frequency_Hz"] if d else None
+        for r, d in zip(rows, dom, strict=True)
+    ]
     ax_f.plot(
         [v for v, f in zip(speeds, freq, strict=True) if f],
         [f for f in freq if f],
@@ -479,6 +510,17 @@ def speed_map_figure(rows: list[dict], modes_hz: Mapping[str, float]):
     ax_f.set_ylabel("frequency [Hz]")
     ax_f.legend(fontsize=7)
     ax_f.set_title("frequency of the dominant growing order", fontsize=9)
+    ratio = [r["rms_m"][-1] / r["rms_m"][0] for r in rows]
+    ax_r.semilogy(speeds, ratio, "o-", color="k")
+    ax_r.axhline(1.0, color="0.5", lw=1)
+    for v, q, r in zip(speeds, ratio, rows, strict=True):
+        ax_r.annotate(r["growth_kind"], (v, q), fontsize=6, rotation=30)
+    ax_r.set_xlabel("speed [km/h]")
+    ax_r.set_ylabel("RMS out-of-roundness, last / first [-]")
+    km = max((r["mileage_km"][-1] for r in rows), default=0.0)
+    ax_r.set_title(
+        f"growth of the whole defect over up to {km:g} km (a loop stops at 0.5 mm)", fontsize=9
+    )
     return fig
 
 
@@ -581,6 +623,7 @@ def summary(numbers: Mapping) -> dict:
             "mileage_km": c["mileage_km"][-1],
             "stopped_by": c["stopped_by"],
             "peak_ratio": [c["peak_ratio"][0], c["peak_ratio"][-1]],
+            "rms_m": [c["rms_m"][0], c["rms_m"][-1]],
             "peak_to_peak_m": [c["peak_to_peak_m"][0], c["peak_to_peak_m"][-1]],
             "median_rate_per_km": c["median_rate_per_km"],
             "coverage": c["coverage"],
@@ -593,6 +636,7 @@ def summary(numbers: Mapping) -> dict:
             "frequency_Hz": r["dominant_growing_order"]["frequency_Hz"],
             "median_rate_per_km": r["median_rate_per_km"],
             "growing_orders_share": r["growing_orders_share"],
+            "rms_ratio": r["rms_m"][-1] / r["rms_m"][0],
             "growth_kind": r["growth_kind"],
         }
         for r in numbers["speed_map"]

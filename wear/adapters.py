@@ -216,7 +216,10 @@ class RunSettings:
     transient_revolutions: float = 0.25  #: revolutions discarded at the start of a run [-]
     warmup: float = 1.0  #: discarded warm-up before a condition's first run [s]
     margin: float = 0.03  #: extra simulated share (rolling radius, creepage) [-]
-    solver: object = None  #: bogie_models.params.SolverSettings; None: RK44, h = 1e-4 s
+    #: bogie_models.params.SolverSettings; None: RK44 at h = 1e-4 s, or at 1e-4 s / k
+    #: where the model's fastest mode needs it (:func:`bogie_models.stable_solver`: low
+    #: speeds, where the creep damping ~ 1/V makes the longitudinal modes fast)
+    solver: object = None
 
     def __post_init__(self):
         for name in ("revolutions",):
@@ -347,6 +350,8 @@ class _AdapterBase:
             )
         if entry is None:
             sim = self._build(condition)
+            if self.settings.solver is None:
+                sim.solver = _bm("stable_solver")(sim.fastest_mode(), sim.solver)
             self._sims[key] = (condition, sim, self._version)
             return sim
         sim = entry[1]
@@ -385,13 +390,14 @@ class _AdapterBase:
         if key not in self._states:
             start = None
             if self.settings.warmup > 0.0:
-                res = sim.run(self.settings.warmup, initial=None, solver=self._solver())
+                res = sim.run(self.settings.warmup, initial=None, solver=sim.solver)
                 start = self._end_state(sim, res)
                 info["warmup_s"] = self.settings.warmup
         else:
             start = self._initial_from(self._states[key])
         duration, discard = self.settings.durations(condition.speed, self._R0())
-        res = sim.run(duration, initial=start, solver=self._solver())
+        res = sim.run(duration, initial=start, solver=sim.solver)
+        info["solver"] = sim.solver.to_dict()
         self._states[key] = self._state_arrays(self._end_state(sim, res))
         series = tuple(
             trim_to_revolutions(s, self.settings.revolutions, float(s.t[0]) + discard)

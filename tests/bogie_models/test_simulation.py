@@ -383,3 +383,23 @@ def test_result_carries_impacts_losses_binned_energy_and_provenance():
     assert s["versions"]["exudyn"].startswith("1.13")
     assert r.parameters["model"]["sprung_mass"] == 9500.0
     assert r.parameters["laws"]["tangential"] == "kalker-she"
+
+
+def test_stable_solver_divides_the_default_step_by_the_smallest_stable_integer():
+    from bogie_models.simulation import STABLE_STEP_FACTOR, stable_solver
+
+    h0 = SolverSettings.default().step
+    lam_edge = STABLE_STEP_FACTOR / h0  # |lambda| h0 exactly at the limit: accepted
+    assert stable_solver(lam_edge).step == h0
+    assert stable_solver(0.0).step == h0
+    assert stable_solver(lam_edge * 1.0001).step == pytest.approx(h0 / 2, rel=1e-15)
+    assert stable_solver(lam_edge * 3.5).step == pytest.approx(h0 / 4, rel=1e-15)
+    for lam in (lam_edge * 1.0001, lam_edge * 3.5, lam_edge * 17.3):
+        s = stable_solver(lam)
+        k = round(h0 / s.step)
+        assert lam * s.step <= STABLE_STEP_FACTOR < lam * h0 / (k - 1)
+    dopri = SolverSettings.reference()
+    assert stable_solver(1e9, dopri) is dopri
+    for bad in (math.nan, -1.0, math.inf):
+        with pytest.raises(ParameterError, match="lam"):
+            stable_solver(bad)

@@ -74,23 +74,43 @@ def test_peak_ratio_and_coverage_on_known_shapes():
     assert math.isnan(we.coverage(around, None))
 
 
-def _row(v, kind, rate, largest):
+def _row(v, kind, rate, largest, rms=(1.0, 2.0)):
     rates = [None] + [largest] + [-1e-4] * 78
     return {
         "speed_kmh": v,
         "growth_kind": kind,
         "dominant_growing_order": {"rate_per_km": rate},
         "growth_rate_per_km": rates,
+        "rms_m": list(rms),
     }
 
 
-def test_growth_kind_by_the_share_of_growing_orders():
-    def numbers(order, share):
-        return {"dominant_growing_order": {"order": order}, "growing_orders_share": share}
+def test_growth_kind_by_the_share_of_growing_orders_and_the_rms():
+    def numbers(order, share, rms=(1.0, 2.0)):
+        return {
+            "dominant_growing_order": {"order": order},
+            "growing_orders_share": share,
+            "rms_m": list(rms),
+        }
 
     assert we.growth_kind(numbers(None, 0.0)) == "none"
     assert we.growth_kind(numbers(22, 0.2)) == "selective"
+    assert we.growth_kind(numbers(22, 0.2, rms=(2.0, 1.0))) == "selective"  # polygon wins
     assert we.growth_kind(numbers(30, 0.9)) == "broadband"
+    assert we.growth_kind(numbers(30, 0.9, rms=(2.0, 1.9))) == "rounds off"
+
+
+def test_rms_out_of_roundness_is_parseval_of_the_harmonics():
+    # RMS of the deviation from the mean radius, sampled, against sqrt(sum A^2 / 2)
+    shape = rounded_flat(we.R0, 0.03)
+    phi = 2 * np.pi * np.arange(4096) / 4096
+    u = shape.u(phi)
+    rms = float(np.sqrt(np.mean((u - u.mean()) ** 2)))
+    amp = shape.harmonics(400).amplitude  # a 30 mm flat has ~1e-4 of its energy above
+    assert we.rms_out_of_roundness(amp) == pytest.approx(rms, rel=1e-3)
+    assert we.rms_out_of_roundness(polygon(we.R0, 12, 1e-5).harmonics(20).amplitude) == (
+        pytest.approx(1e-5 / math.sqrt(2), rel=1e-9)
+    )
 
 
 def test_case_choice_follows_the_map():
@@ -98,13 +118,16 @@ def test_case_choice_follows_the_map():
         _row(40, "broadband", 3e-3, 3e-3),
         _row(100, "selective", 9e-4, 9e-4),
         _row(140, "selective", 6e-4, 6e-4),
-        _row(300, "none", None, -1e-5),
-        _row(250, "none", None, -5e-5),
+        _row(300, "none", None, -1e-5, rms=(1.0, 0.95)),
+        _row(250, "none", None, -5e-5, rms=(1.0, 0.9)),
+        _row(10, "rounds off", 1e-4, 1e-4, rms=(1.0, 0.97)),
     ]
     c = we.choose_cases(rows)
     assert c["polygon"] == 100  # the fastest selective growth, not the broadband 40
-    assert c["contrast"] == 250 and c["contrast_kind"] == "no growth"
+    # of the speeds without growth, the one whose out-of-roundness falls fastest
+    assert c["contrast"] == 250 and c["contrast_kind"] == "no growth (none)"
     assert not c["every_speed_grows"]
+    assert we.choose_cases(rows[:3] + rows[5:])["contrast_kind"] == "no growth (rounds off)"
     every = we.choose_cases(rows[:3])
     assert every["every_speed_grows"] and every["contrast"] == 140
     assert every["contrast_kind"].startswith("slowest growth")

@@ -160,3 +160,29 @@ def test_restored_adapter_continues_exactly():
         y = np.asarray(getattr(again.series[0], name))
         assert x.tobytes() == y.tobytes(), name
     assert "warmup_s" not in again.info  # continued, not warmed up again
+
+
+def test_low_speed_gets_a_stable_step_from_the_creep_mode():
+    # At low speed the fastest mode is the creep mode of a wheelset: creep force
+    # F = -k v_s / V_ref with Kalker's k = G a b C11 per wheel (two wheels on the
+    # wheelset), acting on the wheelset's travel (mass m) and spin (inertia J):
+    #   d v_s / dt = -(2 k / V_ref) (1/m + R0^2 / J) v_s,  V_ref = hypot(V, v0).
+    # At 10 km/h that is 1.7e4 1/s: RK44 at 1e-4 s would be unstable, so the adapter
+    # (no solver given) halves the step.  1 % allows the coupling of the creep mode to
+    # the primary suspension and the pitch of the frame (the rest of the linearisation).
+    from bogie_models.simulation import STABLE_STEP_FACTOR
+
+    p = passenger_bogie()
+    v = 10.0 / 3.6
+    ad = BogieAdapter(p, [FlatRail()], settings=RunSettings(revolutions=1.0, warmup=0.2))
+    ad.set_profiles([ROUND, ROUND])
+    sim = ad.simulation(OperatingCondition("slow", 1.0, v, p.wheel_load, traction=5000.0))
+    laws = sim.model.wheels[0].kernel.laws
+    a, b = laws.semi_axes(p.wheel_load)
+    k = laws.shear_modulus * a * b * laws.c11
+    ws = p.wheelset
+    lam = 2.0 * k / math.hypot(v, laws.creep_speed) * (1 / ws.mass + R0**2 / ws.spin_inertia)
+    assert sim.fastest_mode() == pytest.approx(lam, rel=1e-2)
+    assert lam * 1e-4 > STABLE_STEP_FACTOR  # the default step is refused here ...
+    assert sim.solver.step == pytest.approx(5e-5, rel=1e-12)  # ... half of it is not
+    assert lam * sim.solver.step <= STABLE_STEP_FACTOR
