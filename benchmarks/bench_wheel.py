@@ -12,7 +12,10 @@ Kalker-SHE creep, order-20 polygon of 0.1 mm, 100 km/h, constant-speed guidance
    compiled contact law costs before its first line).
 2. Wall time for 1 s simulated vs. SciPy ``solve_ivp`` on the same equations and
    kernel, at equal accuracy (max normal-force error <= 0.5 % of the static load
-   against a DOP853 rtol 1e-10 reference): the fastest SciPy setting that reaches it.
+   against a DOP853 rtol 1e-10 reference): the fastest setting on each side that
+   reaches it reliably -- it and every tighter setting of its method tried stay under
+   the limit (the impacts make adaptive methods' errors jump with the tolerance); the
+   cheapest setting under the limit at all (luck included) is reported beside it.
 3. Peak memory (RSS) of a 10 s run with full recording, in a fresh process.
 
 Usage: ``python benchmarks/bench_wheel.py [--quick]``; the last line of the output is
@@ -52,6 +55,7 @@ from contact.rail import FlatRail
 R0 = 0.46
 V = 100.0 / 3.6
 H = 1e-4
+LIMIT = 0.005  #: equal accuracy: max normal-force error over the static load [-]
 
 
 def case():
@@ -226,8 +230,7 @@ def scipy_comparison(duration: float) -> dict:
             }
         )
     scipy = []
-    # a ladder fine enough that the cheapest setting under 0.5 % is not a coin toss
-    # (RK45 at rtol 1e-4 lands within 1 % of the limit)
+    # ladders from loose to tight, fine enough to see where each method gets reliable
     for method, rtols in (
         ("RK23", (1e-4, 5e-5, 2e-5)),
         ("RK45", (3e-4, 2e-4, 1e-4, 7e-5, 5e-5, 3e-5, 1e-5)),
@@ -259,17 +262,34 @@ def scipy_comparison(duration: float) -> dict:
             )
     # the settings that reach the accuracy are timed twice more: wall time = median of 3
     for row in exudyn + scipy:
-        if row["error"] <= 0.005:
+        if row["error"] <= LIMIT:
             row["walls_s"] += [row["run"](), row["run"]()]
     for row in exudyn + scipy:
         del row["run"]
         row["wall_s"] = float(np.median(row["walls_s"]))
 
     def cheapest(rows):
-        ok = [r for r in rows if r["error"] <= 0.005]
+        ok = [r for r in rows if r["error"] <= LIMIT]
         return min(ok, key=lambda r: r["wall_s"]) if ok else None
 
-    ex, sp = cheapest(exudyn), cheapest(scipy)
+    def reliable(rows, method):
+        # a setting a user can rely on: it meets the accuracy and so does every tighter
+        # setting of the same method (the ladders run from loose to tight).  Adaptive
+        # methods are not monotone here -- the impacts make the force error jump with the
+        # step sequence (RK45: 0.50, 0.75, 0.31, 1.23, 0.22 % at rtol 1e-4 ... 1e-5) --
+        # so a setting that gets under 0.5 % by luck is not "equal accuracy".
+        ladders: dict = {}
+        for r in rows:
+            ladders.setdefault(r[method], []).append(r)
+        return [
+            r
+            for ladder in ladders.values()
+            for i, r in enumerate(ladder)
+            if all(x["error"] <= LIMIT for x in ladder[i:])
+        ]
+
+    ex, sp = cheapest(reliable(exudyn, "solver")), cheapest(reliable(scipy, "method"))
+    ex_any, sp_any = cheapest(exudyn), cheapest(scipy)
     return {
         "default_wall_s": default.wall_time,
         "default_error": error(default.t, default.normal_force),
@@ -280,6 +300,11 @@ def scipy_comparison(duration: float) -> dict:
         "exudyn_chosen": ex,
         "scipy_chosen": sp,
         "speedup": (sp["wall_s"] / ex["wall_s"]) if (ex and sp) else None,
+        "exudyn_cheapest_any": ex_any,
+        "scipy_cheapest_any": sp_any,
+        "speedup_cheapest_any": (sp_any["wall_s"] / ex_any["wall_s"])
+        if (ex_any and sp_any)
+        else None,
         "speedup_default_vs_scipy": (sp["wall_s"] / default.wall_time) if sp else None,
     }
 
@@ -337,8 +362,12 @@ def main(argv=None) -> dict:
         f"user-function contact can cost); wheel / compiled spring "
         f"{costs['wheel'] / costs['numba']:.2f}"
     )
-    print(f"equal accuracy (<= 0.5 %): Exudyn {cmp['exudyn_chosen']}")
-    print(f"equal accuracy (<= 0.5 %): SciPy {cmp['scipy_chosen']}")
+    print(f"equal accuracy (<= 0.5 %, reliably): Exudyn {cmp['exudyn_chosen']}")
+    print(f"equal accuracy (<= 0.5 %, reliably): SciPy {cmp['scipy_chosen']}")
+    print(
+        f"cheapest under 0.5 % at all (luck included): Exudyn {cmp['exudyn_cheapest_any']}, "
+        f"SciPy {cmp['scipy_cheapest_any']}: {cmp['speedup_cheapest_any']:.2f}x"
+    )
     print(f"default RK44 h = 1e-4: {cmp['default_wall_s']:.3f} s, error {cmp['default_error']:.2e}")
     print(f"memory of the long run: {mem}")
     result = {
@@ -347,6 +376,7 @@ def main(argv=None) -> dict:
         "spring_element_vs_floor_ratio": costs["numba"] / costs["floor"],
         "step_cost_vs_spring_element_ratio": costs["wheel"] / costs["numba"],
         "speedup_vs_scipy": cmp["speedup"],
+        "speedup_vs_scipy_cheapest_any": cmp["speedup_cheapest_any"],
         "max_normal_force_error_vs_reference": cmp["default_error"],
         "peak_memory_mb": mem["peak_mb"],
         "peak_memory_increase_mb": mem["peak_mb"] - mem["before_run_mb"],

@@ -17,15 +17,17 @@ carries no reference values in Exudyn).
 Cost
 ----
 Exudyn passes ``q`` and ``q_t`` as Python lists and calls the function 4 times per
-RK44 step.  Everything the kernel reads is packed into one float64 array (the
-"blob"), so a call is: Python wrapper -> one numba dispatch with seven floats and
-one array -> kernel; the forces come back as a tuple (measured cheaper than
-returning an array, which Exudyn must convert).  Measured per RK44 step
-(``benchmarks/bench_wheel.py``, prototype wheel, 2 shared cores): the same model
-with a C++ linear spring instead of the contact 1.7 us; + Exudyn's four calls of a
-Python function 2.0 us; + four numba dispatches 1.3 us; + the kernel and this
-wrapper 4.7 us (kernel alone 0.77 us a call): 9.6 us in all, 5.7x the floor.  The
-callback and dispatch alone already cost 2.9x the floor.
+RK44 step (counted).  Everything the kernel reads is packed into one float64 array
+(the "blob"), and the user function calls the compiled :func:`element_force` through
+its entry point (:func:`direct_entry`), skipping numba's type dispatch; the forces come
+back as a tuple (measured cheaper than returning an array, which Exudyn must convert).
+Measured per RK44 step (``benchmarks/bench_wheel.py``, prototype wheel, 2 shared
+cores, medians): the same model with a C++ linear spring instead of the contact
+1.78 us (the floor); the contact element with an empty Python body 3.84 us (2.15x:
+Exudyn's four callbacks alone); with a linear spring through this element's compiled
+call path 4.57 us (2.56x); the wheel-rail contact 9.41 us (5.3x; the kernel 0.68 us
+a call).  No Python user-function contact can get under about 2.2x the floor in
+Exudyn 1.13.
 
 Swapping the radius function
 ----------------------------

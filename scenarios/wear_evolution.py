@@ -98,7 +98,7 @@ class CaseSettings:
 
 
 FULL_CASE = CaseSettings(revolutions=6.0, total_distance=3000e3, max_steps=40, adaptive=True)
-FULL_SWEEP = CaseSettings(revolutions=4.0, total_distance=1000e3, max_steps=10, adaptive=False)
+FULL_SWEEP = CaseSettings(revolutions=4.0, total_distance=3000e3, max_steps=20, adaptive=True)
 QUICK_CASE = CaseSettings(revolutions=2.0, total_distance=800e3, max_steps=6, adaptive=False)
 QUICK_SWEEP = CaseSettings(revolutions=2.0, total_distance=600e3, max_steps=4, adaptive=False)
 
@@ -260,11 +260,16 @@ def peak_ratio(amplitude: np.ndarray) -> float:
     return float(a.max() / np.median(a))
 
 
-def rms_out_of_roundness(amplitude) -> float:
-    """RMS of the radius deviation from its mean, from the harmonic amplitudes ``A_n``
-    (orders 1, 2, ...): ``sqrt(sum A_n^2 / 2)`` (Parseval). [m]"""
-    a = np.asarray(amplitude, dtype=float)
-    return float(np.sqrt(0.5 * np.sum(a * a)))
+def rms_out_of_roundness(values) -> float:
+    """RMS of the radius deviation from its mean, from samples of ``u`` on a uniform
+    grid of the circumference (all orders the samples hold). [m]
+
+    Equal to ``sqrt(sum A_n^2 / 2)`` of the harmonic amplitudes (Parseval); the
+    samples are used because the recorded spectrum stops at :data:`MAX_ORDER`, and a
+    flat that rounds off loses most of its RMS above it.
+    """
+    u = np.asarray(values, dtype=float)
+    return float(np.sqrt(np.mean((u - u.mean()) ** 2)))
 
 
 def case_numbers(history: WearHistory, speed_kmh: float) -> dict:
@@ -285,7 +290,9 @@ def case_numbers(history: WearHistory, speed_kmh: float) -> dict:
         "radius_loss_m": history.radius_loss[:, 0].tolist(),
         "peak_to_peak_m": np.ptp(history.values[:, 0, :], axis=1).tolist(),
         "peak_ratio": [peak_ratio(a) for a in amp],
-        "rms_m": [rms_out_of_roundness(a) for a in amp],
+        "rms_m": [rms_out_of_roundness(u) for u in history.values[:, 0, :]],
+        "largest_gain": float(np.max(amp[-1, lo - 1 : hi] / amp[0, lo - 1 : hi])),
+        "largest_gain_order": int(np.argmax(amp[-1, lo - 1 : hi] / amp[0, lo - 1 : hi]) + lo),
         "dominant_growing_order": dom.to_dict(),
         "growth_rate_per_km": fit.to_dict()["rate_per_km"],
         "growing_orders_share": float(np.mean(rates > 0.0)),
@@ -297,28 +304,42 @@ def case_numbers(history: WearHistory, speed_kmh: float) -> dict:
     }
 
 
+#: An order grows when its amplitude at least doubles over the loop. [-]
+GROWTH_GAIN = 2.0
+
+
 def growth_kind(numbers: Mapping) -> str:
-    """How the out-of-roundness evolves over a loop (orders 2..60 of the flat wheel).
+    """How the out-of-roundness of the flat wheel evolves over a loop (orders 2..60).
 
-    * ``"none"`` -- no order grows significantly (:func:`wear.growth.dominant_growing_order`);
-    * ``"selective"`` -- a band grows while most orders decay: a polygonal pattern
-      grows and the flat itself rounds off;
-    * ``"rounds off"`` -- most orders change alike and the RMS out-of-roundness
-      (:func:`rms_out_of_roundness`) falls: the flat gets shallower and longer, its
-      spectrum narrows towards the low orders (whose amplitudes may rise a little), and
-      no band takes over;
-    * ``"broadband"`` -- most orders grow and the RMS out-of-roundness rises: the
-      defect deepens as a whole.
+    An order *grows* when its amplitude at least doubles over the loop (last over
+    first step, :data:`GROWTH_GAIN`), and it must be a significant growing order
+    (:func:`wear.growth.dominant_growing_order`).  The actual gain is used, not the
+    fitted rate extrapolated: a flat that spreads lifts its low orders quickly at
+    first and then ever more slowly (at 10 km/h: 2.6e-4/km over the first 300 km,
+    7.5e-5/km over 3000 km) -- that is not exponential growth.  Then:
 
-    "Most" is more than half of the orders (no tuned threshold).  ``"none"`` and
-    ``"rounds off"`` are the speeds where the flat does not grow (:data:`NOT_GROWING`).
+    * ``"selective"`` -- an order grows and fewer than half of the orders have a
+      positive rate: a band takes over, a polygonal pattern grows;
+    * ``"broadband"`` -- an order grows and most orders rise: the defect deepens;
+    * ``"rounds off"`` -- no order grows and the RMS out-of-roundness over all orders
+      (:func:`rms_out_of_roundness`) falls: the wear takes the flat away (a band may
+      still rise underneath, too slowly to double: its rate is reported);
+    * ``"none"`` -- no order grows, and the RMS does not fall.
+
+    ``"none"`` and ``"rounds off"`` are the speeds where the flat does not grow
+    (:data:`NOT_GROWING`).  The RMS alone would not do: at 200 km/h the flat's own decay
+    outweighs the order-10 band over the first 2000 km (RMS 0.66x at 2200 km) before
+    the polygon takes over (1.13x at 3000 km).  The answer depends on the mileage
+    studied, as any "does not grow" of a linear feedback must.
     """
-    if numbers["dominant_growing_order"]["order"] is None:
-        return "none"
-    if numbers["growing_orders_share"] < 0.5:
-        return "selective"
-    rms = numbers["rms_m"]
-    return "rounds off" if rms[-1] < rms[0] else "broadband"
+    grows = (
+        numbers["dominant_growing_order"]["order"] is not None
+        and numbers["largest_gain"] >= GROWTH_GAIN
+    )
+    if not grows:
+        rms = numbers["rms_m"]
+        return "rounds off" if rms[-1] < rms[0] else "none"
+    return "selective" if numbers["growing_orders_share"] < 0.5 else "broadband"
 
 
 #: Kinds of :func:`growth_kind` in which the flat does not grow.
@@ -345,8 +366,10 @@ def coverage(values, order: int | None, half_width: int = 3) -> float:
 def choose_cases(rows: list[dict]) -> dict:
     """The two speeds the scenario shows, chosen from the speed map (not fixed in code).
 
-    ``polygon``: of the speeds with selective growth (:func:`growth_kind`), the one with
-    the fastest dominant growth (any growing speed if none is selective).
+    ``polygon``: of the speeds with selective growth (:func:`growth_kind`), the most
+    selective one -- the smallest share of growing orders, i.e. the band grows while
+    nearly all other orders decay (ties: the faster dominant growth); any growing speed,
+    fastest dominant growth first, if none is selective.
     ``contrast``: a speed where the flat does not grow (:data:`NOT_GROWING`) if the map
     has one -- the one whose RMS out-of-roundness falls fastest; otherwise the speed
     where the dominant order grows slowest, and ``every_speed_grows`` is True -- the
@@ -365,11 +388,14 @@ def choose_cases(rows: list[dict]) -> dict:
     selective = [r for r in rows if r["growth_kind"] == "selective"]
     growing = [r for r in rows if r["growth_kind"] not in NOT_GROWING]
     calm = [r for r in rows if r["growth_kind"] in NOT_GROWING]
-    pool = selective or growing
+    if selective:
+        polygon = min(selective, key=lambda r: (r["growing_orders_share"], -rate(r)))
+    else:
+        polygon = max(growing, key=rate) if growing else None
     out = {
         "every_speed_grows": not calm,
         "kinds": dict(zip([f"{r['speed_kmh']:g}" for r in rows], kinds, strict=True)),
-        "polygon": max(pool, key=rate)["speed_kmh"] if pool else None,
+        "polygon": polygon["speed_kmh"] if polygon else None,
     }
     if calm:
         best = min(calm, key=rms_change)
@@ -552,6 +578,7 @@ def run(out_dir, quick: bool = False) -> dict:
             "traction_per_wheel_N": TRACTION,
             "wear_law": EnergyLaw.usfd_mild().to_dict(),
             "case_settings": case.__dict__,
+            "growth_gain": GROWTH_GAIN,
             "sweep_settings": sweep_case.__dict__,
         },
     }

@@ -74,56 +74,62 @@ def test_peak_ratio_and_coverage_on_known_shapes():
     assert math.isnan(we.coverage(around, None))
 
 
-def _row(v, kind, rate, largest, rms=(1.0, 2.0)):
+def _row(v, kind, rate, largest, rms=(1.0, 2.0), share=0.3):
     rates = [None] + [largest] + [-1e-4] * 78
     return {
         "speed_kmh": v,
         "growth_kind": kind,
+        "growing_orders_share": share,
         "dominant_growing_order": {"rate_per_km": rate},
         "growth_rate_per_km": rates,
         "rms_m": list(rms),
     }
 
 
-def test_growth_kind_by_the_share_of_growing_orders_and_the_rms():
-    def numbers(order, share, rms=(1.0, 2.0)):
+def test_growth_kind_by_doubling_over_the_loop_then_share_or_rms():
+    def numbers(order, gain, share, rms=(1.0, 2.0)):
         return {
             "dominant_growing_order": {"order": order},
+            "largest_gain": gain,
             "growing_orders_share": share,
             "rms_m": list(rms),
         }
 
-    assert we.growth_kind(numbers(None, 0.0)) == "none"
-    assert we.growth_kind(numbers(22, 0.2)) == "selective"
-    assert we.growth_kind(numbers(22, 0.2, rms=(2.0, 1.0))) == "selective"  # polygon wins
-    assert we.growth_kind(numbers(30, 0.9)) == "broadband"
-    assert we.growth_kind(numbers(30, 0.9, rms=(2.0, 1.9))) == "rounds off"
+    assert we.growth_kind(numbers(22, 2.0, 0.2)) == "selective"  # doubled: grows
+    assert we.growth_kind(numbers(22, 8.0, 0.2, rms=(2.0, 1.0))) == "selective"
+    assert we.growth_kind(numbers(30, 3.0, 0.9)) == "broadband"
+    # not doubled: the wheel gets rounder, or stays as it is
+    assert we.growth_kind(numbers(27, 1.99, 0.4, rms=(2.0, 1.9))) == "rounds off"
+    assert we.growth_kind(numbers(27, 1.99, 0.4, rms=(2.0, 2.1))) == "none"
+    assert we.growth_kind(numbers(None, 5.0, 0.0, rms=(2.0, 1.0))) == "rounds off"
 
 
 def test_rms_out_of_roundness_is_parseval_of_the_harmonics():
-    # RMS of the deviation from the mean radius, sampled, against sqrt(sum A^2 / 2)
-    shape = rounded_flat(we.R0, 0.03)
+    # RMS of the sampled deviation from the mean radius against sqrt(sum A^2 / 2):
+    # a polygon's is A / sqrt(2) exactly; a 30 mm flat's harmonics up to order 400 hold
+    # all but ~1e-3 of it (its spectrum decays beyond 2 pi R0 / L ~ 100)
     phi = 2 * np.pi * np.arange(4096) / 4096
-    u = shape.u(phi)
-    rms = float(np.sqrt(np.mean((u - u.mean()) ** 2)))
-    amp = shape.harmonics(400).amplitude  # a 30 mm flat has ~1e-4 of its energy above
-    assert we.rms_out_of_roundness(amp) == pytest.approx(rms, rel=1e-3)
-    assert we.rms_out_of_roundness(polygon(we.R0, 12, 1e-5).harmonics(20).amplitude) == (
-        pytest.approx(1e-5 / math.sqrt(2), rel=1e-9)
+    assert we.rms_out_of_roundness(polygon(we.R0, 12, 1e-5).u(phi)) == pytest.approx(
+        1e-5 / math.sqrt(2), rel=1e-9
     )
+    shape = rounded_flat(we.R0, 0.03)
+    amp = shape.harmonics(400).amplitude
+    parseval = math.sqrt(0.5 * float(np.sum(amp**2)))
+    assert we.rms_out_of_roundness(shape.u(phi)) == pytest.approx(parseval, rel=1e-3)
 
 
 def test_case_choice_follows_the_map():
     rows = [
-        _row(40, "broadband", 3e-3, 3e-3),
-        _row(100, "selective", 9e-4, 9e-4),
-        _row(140, "selective", 6e-4, 6e-4),
+        _row(40, "broadband", 3e-3, 3e-3, share=0.9),
+        _row(100, "selective", 9e-4, 9e-4, share=0.4),
+        _row(140, "selective", 6e-4, 6e-4, share=0.2),
         _row(300, "none", None, -1e-5, rms=(1.0, 0.95)),
         _row(250, "none", None, -5e-5, rms=(1.0, 0.9)),
         _row(10, "rounds off", 1e-4, 1e-4, rms=(1.0, 0.97)),
     ]
     c = we.choose_cases(rows)
-    assert c["polygon"] == 100  # the fastest selective growth, not the broadband 40
+    # the most selective growth (fewest growing orders), not the faster 100 or 40
+    assert c["polygon"] == 140
     # of the speeds without growth, the one whose out-of-roundness falls fastest
     assert c["contrast"] == 250 and c["contrast_kind"] == "no growth (none)"
     assert not c["every_speed_grows"]
@@ -199,3 +205,21 @@ def test_wear_job_names_unsupported_keys(tmp_path):
     data = config.load(path).to_dict()
     with pytest.raises(ScenarioError, match=r"run\.drive_torque"):
         we.wear_setup(data, "bad.toml")
+
+
+def test_at_10_kmh_the_flat_rounds_off_and_at_20_kmh_it_deepens():
+    # The speed map's two low-speed regimes on short loops (2 revolutions a run, 3 steps
+    # of 100 km).  At 10 km/h the wheel stays on the rail over the flat (measured
+    # minimum normal force 9.4 kN of 54.5 kN): the flat wears shallower and longer, no
+    # band grows -- a speed where it does not grow.  From 12 km/h on it leaves the rail
+    # (minimum 0 N) and, under 5 kN of traction, the slip around the landing
+    # concentrates the frictional work on the flat: it deepens (the map: RMS x 8 over
+    # 800 km at 15 km/h).  The signs are the claim; each step must go the same way.
+    short = we.CaseSettings(revolutions=2.0, total_distance=300e3, max_steps=3, adaptive=False)
+    slow = we.case_numbers(we.wear_case(10.0, short), 10.0)
+    fast = we.case_numbers(we.wear_case(20.0, short), 20.0)
+    assert np.all(np.diff(slow["rms_m"]) < 0.0)
+    assert np.all(np.diff(slow["peak_to_peak_m"]) < 0.0)
+    assert we.growth_kind(slow) in we.NOT_GROWING
+    assert np.all(np.diff(fast["rms_m"]) > 0.0)
+    assert we.growth_kind(fast) == "broadband"
