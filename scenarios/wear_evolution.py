@@ -19,25 +19,33 @@ wheelset rolling and moving longitudinally on its primary guidance (25-27 Hz, li
 damped).  A wavelength-fixing resonance makes the dominant growing order fall as
 ``1 / V``, at a fixed frequency.
 
-What the model gives (``wear_evolution.json``; measured, not tuned): the P2-type
-ringing after each impact imprints a wave packet in the flat's wake, and its band
-grows at every speed of the map, at 200-215 Hz (1.03-1.11 times the P2 mode) -- order
-33 at 60 km/h down to 9 at 250 km/h.  At 40-80 km/h most orders grow with it (the
-defect deepens as a whole); from 100 km/h on the band grows while the flat itself
-rounds off, ever more slowly with speed over the map's first 1000 km (about 1e-3/km
-at 100 km/h, 2e-4/km at 200-250 km/h).  No speed without growth was found in
-40-250 km/h.  Over 3000 km at 200 km/h the flat rounds off (0.12 -> 0.06 mm peak to
-peak) while order 10 (192 Hz) takes over the spectrum: the flat turns into a polygon.
+What the model gives (``wear_evolution.json``; measured, not tuned; "grows" = an
+order at least doubles over the loop, :func:`growth_kind`; loops of up to 3000 km):
+
+* 10 km/h -- the flat does not grow.  The wheel stays on the rail over it (minimum
+  normal force 9.4 kN of 54.5 kN); the flat wears shallower and longer (depth 122 ->
+  83 um, RMS out-of-roundness x0.82 over 3000 km), and no order doubles: the fastest,
+  order 27 -- 26 Hz, the rolling-longitudinal mode (25.5 Hz) -- rises x1.28.
+* 15-40 km/h -- the flat deepens as a whole (RMS x1.8-5.3 within 400 km).  From
+  12 km/h on the wheel leaves the rail over the flat, and under traction the
+  frictional power around the landing peaks at 30-80 times its median.
+* 60-250 km/h -- the P2-type ringing after each impact imprints a wave packet in the
+  flat's wake, and its band grows at 192-215 Hz (0.99-1.11 times the P2 mode): order
+  37 at 60 km/h down to 8 at 250 km/h.  From 200 km/h on the flat itself rounds off
+  while the band takes over the whole wheel: over 3000 km at 200 km/h the peak to
+  peak falls 0.12 -> 0.06 mm and order 10 (192 Hz) grows x7.4 (largest/median
+  harmonic 1.07 -> 20.7): the flat turns into a polygon.
 
 ``run(out_dir, quick=False)`` writes into ``out_dir``:
 
 * ``evolution_<V>kmh.png`` -- paper Fig. 12 style: polar plot of the flat wheel's
   radius over mileage (deviation magnified), waterfall of its order spectrum, and the
   amplitude of the fastest orders over mileage, for two speeds chosen from the speed
-  map (:func:`choose_cases`): the fastest selective (polygonal) growth, and a speed
+  map (:func:`choose_cases`): the most selective (polygonal) growth, and a speed
   without growth -- or, if the map has none, the slowest growth (it says so);
 * ``speed_map.png`` -- growth rate per order over speed; the dominant growing order
-  over speed against ``2 pi R0 f / V`` of the model's modes, and its frequency;
+  over speed against ``2 pi R0 f / V`` of the model's modes, and its frequency; the
+  RMS out-of-roundness at the end of each loop over its start;
 * ``wear_evolution.json`` -- all numbers (modes, expected orders, per-step spectra of
   both cases, growth rates per order and speed, dominant orders and frequencies).
 
@@ -651,6 +659,8 @@ def summary(numbers: Mapping) -> dict:
             "stopped_by": c["stopped_by"],
             "peak_ratio": [c["peak_ratio"][0], c["peak_ratio"][-1]],
             "rms_m": [c["rms_m"][0], c["rms_m"][-1]],
+            "largest_gain": c["largest_gain"],
+            "largest_gain_order": c["largest_gain_order"],
             "peak_to_peak_m": [c["peak_to_peak_m"][0], c["peak_to_peak_m"][-1]],
             "median_rate_per_km": c["median_rate_per_km"],
             "coverage": c["coverage"],
@@ -664,6 +674,9 @@ def summary(numbers: Mapping) -> dict:
             "median_rate_per_km": r["median_rate_per_km"],
             "growing_orders_share": r["growing_orders_share"],
             "rms_ratio": r["rms_m"][-1] / r["rms_m"][0],
+            "largest_gain": r["largest_gain"],
+            "largest_gain_order": r["largest_gain_order"],
+            "mileage_km": r["mileage_km"][-1],
             "growth_kind": r["growth_kind"],
         }
         for r in numbers["speed_map"]
