@@ -23,10 +23,10 @@ its entry point (:func:`direct_entry`), skipping numba's type dispatch; the forc
 back as a tuple (measured cheaper than returning an array, which Exudyn must convert).
 Measured per RK44 step (``benchmarks/bench_wheel.py``, prototype wheel, 2 shared
 cores, medians): the same model with a C++ linear spring instead of the contact
-1.78 us (the floor); the contact element with an empty Python body 3.84 us (2.15x:
+1.77 us (the floor); the contact element with an empty Python body 3.77 us (2.13x:
 Exudyn's four callbacks alone); with a linear spring through this element's compiled
-call path 4.57 us (2.56x); the wheel-rail contact 9.41 us (5.3x; the kernel 0.68 us
-a call).  No Python user-function contact can get under about 2.2x the floor in
+call path 4.57 us (2.58x); the wheel-rail contact 9.18 us (5.18x; the kernel 0.69 us
+a call).  No Python user-function contact can get under about 2.1x the floor in
 Exudyn 1.13.
 
 Swapping the radius function

@@ -70,7 +70,7 @@ from contact.radius import TrigPolynomial
 from contact.rail import FlatRail
 from contact.shapes import rounded_flat
 from wear.adapters import BogieAdapter, RunSettings
-from wear.growth import dominant_growing_order, order_of_frequency
+from wear.growth import DEFAULT_FLOOR, dominant_growing_order, order_of_frequency
 from wear.laws import EnergyLaw
 from wear.loop import (
     AdaptiveStep,
@@ -280,6 +280,23 @@ def rms_out_of_roundness(values) -> float:
     return float(np.sqrt(np.mean((u - u.mean()) ** 2)))
 
 
+def largest_gain(amplitude: np.ndarray, lo: int, hi: int) -> tuple[float, int | None]:
+    """Largest amplitude ratio last / first step over orders ``lo..hi``, and its order.
+
+    ``amplitude`` is (steps, orders from 1); orders absent at the first step (amplitude
+    at or below :data:`wear.growth.DEFAULT_FLOOR`) have no ratio.  (0.0, None) if none
+    has one.
+    """
+    a0 = np.asarray(amplitude)[0, lo - 1 : hi]
+    a1 = np.asarray(amplitude)[-1, lo - 1 : hi]
+    ok = a0 > DEFAULT_FLOOR
+    if not np.any(ok):
+        return 0.0, None
+    g = np.where(ok, a1 / np.where(ok, a0, 1.0), -np.inf)
+    i = int(np.argmax(g))
+    return float(g[i]), i + lo
+
+
 def case_numbers(history: WearHistory, speed_kmh: float) -> dict:
     """Growth, dominant order and spectra of the flat wheel (wheel 0) of one loop."""
     V = speed_kmh / 3.6
@@ -290,6 +307,7 @@ def case_numbers(history: WearHistory, speed_kmh: float) -> dict:
     amp = history.amplitude[:, 0, :]
     lo, hi = FIT_ORDERS
     rates = fit.rate[lo - 1 : hi]
+    gain, gain_order = largest_gain(amp, lo, hi)
     return {
         "speed_kmh": speed_kmh,
         "steps": history.n_steps,
@@ -299,8 +317,8 @@ def case_numbers(history: WearHistory, speed_kmh: float) -> dict:
         "peak_to_peak_m": np.ptp(history.values[:, 0, :], axis=1).tolist(),
         "peak_ratio": [peak_ratio(a) for a in amp],
         "rms_m": [rms_out_of_roundness(u) for u in history.values[:, 0, :]],
-        "largest_gain": float(np.max(amp[-1, lo - 1 : hi] / amp[0, lo - 1 : hi])),
-        "largest_gain_order": int(np.argmax(amp[-1, lo - 1 : hi] / amp[0, lo - 1 : hi]) + lo),
+        "largest_gain": gain,
+        "largest_gain_order": gain_order,
         "dominant_growing_order": dom.to_dict(),
         "growth_rate_per_km": fit.to_dict()["rate_per_km"],
         "growing_orders_share": float(np.mean(rates > 0.0)),

@@ -104,6 +104,15 @@ def test_growth_kind_by_doubling_over_the_loop_then_share_or_rms():
     assert we.growth_kind(numbers(None, 5.0, 0.0, rms=(2.0, 1.0))) == "rounds off"
 
 
+def test_largest_gain_skips_orders_absent_at_the_start():
+    amp = np.zeros((3, 10))
+    amp[0, 1:4] = [1.0, 2.0, 4.0]  # orders 2..4
+    amp[-1, 1:4] = [3.0, 2.0, 1.0]
+    amp[-1, 5] = 7.0  # order 6 appears from nothing: no ratio
+    assert we.largest_gain(amp, 2, 10) == (3.0, 2)
+    assert we.largest_gain(np.zeros((2, 10)), 2, 10) == (0.0, None)
+
+
 def test_rms_out_of_roundness_is_parseval_of_the_harmonics():
     # RMS of the sampled deviation from the mean radius against sqrt(sum A^2 / 2):
     # a polygon's is A / sqrt(2) exactly; a 30 mm flat's harmonics up to order 400 hold
