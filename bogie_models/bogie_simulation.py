@@ -23,7 +23,6 @@ checks for divergence (:class:`~bogie_models.results.DivergenceError`) and retur
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 
 import exudyn as exu
@@ -49,11 +48,6 @@ from bogie_models.vehicles import BogieParams
 from contact.kernel import OUT_FN, OUT_FX, OUT_FY, OUT_PHI, OUT_VSLIP
 
 TWO_PI = 2.0 * math.pi
-
-
-def _exudyn_settings(duration: float, solver: SolverSettings) -> exu.SimulationSettings:
-    """The single-wheel simulation's Exudyn settings (they depend on the solver only)."""
-    return _single.simulation_settings(duration, solver)
 
 
 @dataclass(frozen=True)
@@ -610,20 +604,7 @@ class BogieSimulation:
         initial = initial or eq.state
         self._check_step(solver, eq.state)
         self._set_initial(initial)
-        ss = _exudyn_settings(duration, solver)
-        t0 = time.perf_counter()
-        try:
-            with _single.quiet():
-                ok = self.mbs.SolveDynamic(
-                    ss, solverType=_single._SOLVER_TYPES[solver.method], storeSolver=True
-                )
-        except (exu.SolverError, RuntimeError, ValueError) as err:
-            raise DivergenceError(f"run: Exudyn's {solver.method} solve failed: {err}") from err
-        wall = time.perf_counter() - t0
-        steps = int(self.mbs.sys["dynamicSolver"].it.currentStepIndex)
-        if not ok:
-            raise DivergenceError(f"run: Exudyn's {solver.method} solve reported failure")
-        raw = {k: self.mbs.GetSensorStoredData(s) for k, s in self._sensors.items()}
+        raw, wall, steps = _single.solve(self.mbs, duration, solver, self._sensors)
         info = {
             "solver": solver.to_dict(),
             "equilibrium": {

@@ -177,6 +177,28 @@ def stable_solver(lam: float, base: SolverSettings | None = None) -> SolverSetti
     return base if k == 1 else replace(base, step=base.step / k)
 
 
+def solve(mbs: exu.MainSystem, duration: float, solver: SolverSettings, sensors: dict):
+    """One headless ``SolveDynamic`` of ``duration`` with ``solver``: the sensors' stored
+    data, the wall time [s] and the steps taken.
+
+    Raises :class:`DivergenceError` when Exudyn raises or reports failure (the
+    results' own checks come after, in the caller).
+    """
+    ss = simulation_settings(duration, solver)
+    t0 = time.perf_counter()
+    try:
+        with quiet():
+            ok = mbs.SolveDynamic(ss, solverType=_SOLVER_TYPES[solver.method], storeSolver=True)
+    except (exu.SolverError, RuntimeError, ValueError) as err:
+        raise DivergenceError(f"run: Exudyn's {solver.method} solve failed: {err}") from err
+    wall = time.perf_counter() - t0
+    steps = int(mbs.sys["dynamicSolver"].it.currentStepIndex)
+    if not ok:
+        raise DivergenceError(f"run: Exudyn's {solver.method} solve reported failure")
+    raw = {k: mbs.GetSensorStoredData(s) for k, s in sensors.items()}
+    return raw, wall, steps
+
+
 def simulation_settings(duration: float, solver: SolverSettings) -> exu.SimulationSettings:
     """Exudyn settings of a headless run of ``duration`` with ``solver`` (no files, no output)."""
     ss = exu.SimulationSettings()
@@ -461,20 +483,7 @@ class Simulation:
         self.mbs.systemData.SetODE2Coordinates(q, configuration=exu.ConfigurationType.Initial)
         self.mbs.systemData.SetODE2Coordinates_t(v, configuration=exu.ConfigurationType.Initial)
         self.element.set_warm_angle(initial.contact_angle, initial.wheel_q[2])
-        ss = simulation_settings(duration, solver)
-        t0 = time.perf_counter()
-        try:
-            with quiet():
-                ok = self.mbs.SolveDynamic(
-                    ss, solverType=_SOLVER_TYPES[solver.method], storeSolver=True
-                )
-        except (exu.SolverError, RuntimeError, ValueError) as err:
-            raise DivergenceError(f"run: Exudyn's {solver.method} solve failed: {err}") from err
-        wall = time.perf_counter() - t0
-        steps = int(self.mbs.sys["dynamicSolver"].it.currentStepIndex)
-        if not ok:
-            raise DivergenceError(f"run: Exudyn's {solver.method} solve reported failure")
-        raw = {k: self.mbs.GetSensorStoredData(s) for k, s in self._sensors.items()}
+        raw, wall, steps = solve(self.mbs, duration, solver, self._sensors)
         start = {k: v for k, v in initial.__dict__.items() if not k.startswith("track_")}
         info = {"solver": solver.to_dict(), "initial": start}
         info["equilibrium"] = {
